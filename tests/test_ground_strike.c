@@ -22,6 +22,9 @@
  *   the tips ride at that height plus the beam-theory difference of the tip's and
  *   the skid point's deflections (FEM within 1 %; the 8-segment chain, fast and
  *   all-in-ODE, within 3 % of that difference, and within 0.5 % of each other).
+ * - The lowered boom's run again without the watch (RunOptions.skip_ground_watch, as a
+ *   fit runs it): no strike recorded and every logged value the same to the bit, since
+ *   the watch only reads the motion.
  * - The default scene over 10 s of its track never touches: no event, and its
  *   tips' lowest height is above the ground. */
 #include "check.h"
@@ -42,6 +45,25 @@ int main(void)
         CHECK_REL("lowered boom: speed into the ground (m/s)", g->speed, 0.1, 0.01);
         CHECK_ABS("lowered boom: deepest at the run's end (m), 0.1 m/s x 0.8 s", g->depth, 0.08, 2e-4);
         CHECK_ABS("lowered boom: still in at the run's end (s)", g->t_end, 9.0, 1e-9);
+    }
+    {
+        RunOptions unwatched = run_options_default();
+        unwatched.skip_ground_watch = 1;
+        RunResult u;
+        BsError err = {0, ""};
+        if (run_model(&m, &unwatched, &u, &err)) {
+            FAILF("FAIL lowered boom without the ground watch: %s\n", err.message);
+        } else {
+            CHECK("lowered boom without the ground watch: no strike recorded", u.n_strikes == 0, "%d", u.n_strikes);
+            size_t n = (size_t)r.n_samples * (1 + r.n_channels), differ = 0;
+            if (u.n_samples == r.n_samples && u.n_channels == r.n_channels)
+                for (size_t i = 0; i < n; i++)
+                    differ += u.samples[i] != r.samples[i];
+            CHECK("lowered boom without the ground watch: every logged value the same to the bit",
+                  u.n_samples == r.n_samples && u.n_channels == r.n_channels && differ == 0,
+                  "%d rows against %d, %zu values differ", u.n_samples, r.n_samples, differ);
+            run_result_free(&u);
+        }
     }
     run_result_free(&r);
     model_free(&m);

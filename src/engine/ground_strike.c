@@ -244,3 +244,4 @@ void skid_forces(Sim *sim, int k)
 
 int sim_n_ground_strikes(const Sim *sim) { return sim->n_strikes; }
 const GroundStrike *sim_ground_strikes(const Sim *sim) { return sim->strikes; }
+void sim_watch_ground(Sim *sim, int on) { sim->watch_ground = on != 0; }

@@ -293,6 +293,7 @@ int run_model(const Model *model, const RunOptions *opt, RunResult *r, BsError *
         return rc;
     }
     free(settle.rows);
+    sim_watch_ground(sim, !opt->skip_ground_watch);
     for (int c = 0; c < nc; c++) {
         snprintf(r->names[c], sizeof r->names[c], "%s", sim_channel_name(sim, c));
         snprintf(r->units[c], sizeof r->units[c], "%s", sim_channel_unit(sim, c));

@@ -55,6 +55,8 @@ typedef struct RunOptions {
        caller: sim_rest_free) when not NULL */
     const SimRest *start_rest;
     SimRest *rest_out;
+    int skip_ground_watch;    /* 1: no ground strikes watched (sim_watch_ground), none in
+                                 the result */
 } RunOptions;
 
 RunOptions run_options_default(void);

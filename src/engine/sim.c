@@ -95,7 +95,8 @@ int sim_step(Sim *sim, BsError *err)
     if (!sim->settling) {
         sim->t += sim->model->step;
         sim->steps++;
-        ground_strike_check(sim);
+        if (sim->watch_ground)
+            ground_strike_check(sim);
     }
     return divergence_check(sim, err);
 }
@@ -145,6 +146,7 @@ int sim_create_from(const Model *model, const SimRest *start, SimSampleFn on_sam
     sim->on_settle_sample = on_sample;
     sim->settle_ctx = ctx;
     sim->settle_rate = SETTLE_RATE;
+    sim->watch_ground = 1;
     ALLOC(sim->body, model->n_bodies);
     ALLOC(sim->joint, model->n_joints);
     ALLOC(sim->origin0, model->n_bodies);

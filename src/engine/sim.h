@@ -122,6 +122,10 @@ typedef struct GroundStrike {
 } GroundStrike;
 int sim_n_ground_strikes(const Sim *sim);
 const GroundStrike *sim_ground_strikes(const Sim *sim);
+/* on 0: the strikes are not watched (none recorded; the motion is the same, for the
+ * watch only reads it): a run whose strikes nobody reads (a fit) saves a sixth of a
+ * release test's time. On by default. */
+void sim_watch_ground(Sim *sim, int on);
 
 /* Bodies whose static equilibrium search did not converge (0 = all found). */
 int sim_equilibrium_failed(const Sim *sim);

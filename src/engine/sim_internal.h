@@ -126,6 +126,7 @@ struct Sim {
     int equilibrium_failed;
     int from_rest;             /* 1: the search started from a given rest (sim_create_from) */
     /* ground strikes so far (ground_strike.c) */
+    int watch_ground;          /* 1: ground_strike_check every step (sim_watch_ground) */
     GroundStrike *strikes;
     int n_strikes, cap_strikes;
 };

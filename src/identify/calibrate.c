@@ -4,6 +4,7 @@
 
 #include <cjson/cJSON.h>
 #include <lapacke.h>
+#include <limits.h>
 #include <math.h>
 #include <nlopt.h>
 #include <stdio.h>
@@ -17,6 +18,7 @@
 #define DIVERGED_SSR_PER_RESIDUAL 1e6 /* what a diverged run scores, per residual */
 #define SHIFT_GRID_MAX 40             /* grid intervals of the time-shift search */
 #define GOLDEN_STEPS 30
+#define LM_MAX_STEPS 30               /* Levenberg-Marquardt steps of a fit by that method */
 
 double cal_bic(double ssr, int n, int k)
 {
@@ -466,6 +468,7 @@ static int simulate(Evaluator *e, const double *values, BsError *err)
     SimRest rest = {{0}, 0, NULL};
     ropt.start_rest = rest_predict(e, values);
     ropt.rest_out = &rest;
+    ropt.skip_ground_watch = 1; /* a fit reads the sensors only */
     rc = run_model(&model, &ropt, &e->run, &run_err);
     if (rc == BS_ERR_RUN && ropt.start_rest) {
         /* from the scene's pose, as without a start */
@@ -653,14 +656,19 @@ done:
 }
 
 
-/* Levenberg-Marquardt steps from v (see CalProblem.polish_steps); v and *ssr
+/* Levenberg-Marquardt steps from v (CalProblem.polish_steps and method); v and *ssr
    updated in place. Down a long valley a derivative-free optimiser stops short; a
-   step along the Jacobian goes down it. */
-static int polish(Evaluator *e, const CalParam *params, int n, double *v, double *ssr, int steps,
-                  double *J_out, int *J_at_v, BsError *err)
+   step along the Jacobian goes down it. At most max_steps steps and max_sims
+   simulations (a Jacobian and one trial must fit in what is left). A value on a
+   bound of its scaled range whose gradient pushes it out is held there for the step.
+   Ends when the Gauss-Newton step would move the values by less than 0.1 sigma
+   (du' J'J du < 0.01 s^2) or no trial lowers the SSR: then J_out holds the Jacobian at
+   v (*J_at_v = 1) for the covariance. */
+static int polish(Evaluator *e, const CalParam *params, int n, double *v, double *ssr, int max_steps,
+                  int max_sims, double *J_out, int *J_at_v, BsError *err)
 {
     *J_at_v = 0;
-    int m = e->n_fit * e->p->rec->n_channels;
+    int m = e->n_fit * e->p->rec->n_channels, sims0 = e->sims;
     double *J = malloc((size_t)m * n * sizeof *J);
     double *r0 = malloc((size_t)m * sizeof *r0), *rp = malloc((size_t)m * sizeof *rp);
     int rc = BS_OK;
@@ -669,12 +677,12 @@ static int polish(Evaluator *e, const CalParam *params, int n, double *v, double
         goto done;
     }
     double lambda = 1e-3;
-    for (int it = 0; it < steps; it++) {
+    for (int it = 0; it < max_steps; it++) {
         CalEval ev;
         memset(&ev, 0, sizeof ev);
         if ((rc = evaluate(e, v, 0, r0, &ev, err)))
             goto done;
-        if (ev.status != BS_OK)
+        if (ev.status != BS_OK || e->sims - sims0 + n + 1 > max_sims)
             break;
         double s0 = ev.ssr_fit, u0[CAL_MAX_PARAMS];
         for (int k = 0; k < n; k++) {
@@ -699,18 +707,48 @@ static int polish(Evaluator *e, const CalParam *params, int n, double *v, double
                 A[a * n + b] = A[b * n + a] = sum;
             }
         }
+        /* the free values: not on a bound with the gradient pushing out */
+        int fr[CAL_MAX_PARAMS], nf = 0;
+        for (int k = 0; k < n; k++)
+            if (!((u0[k] <= 0 && g[k] > 0) || (u0[k] >= 1 && g[k] < 0)))
+                fr[nf++] = k;
+        if (nf == 0) {
+            memcpy(J_out, J, (size_t)m * n * sizeof *J);
+            *J_at_v = 1;
+            break;
+        }
+        /* the Gauss-Newton step's size in sigma: converged below 0.1 */
+        double s2 = s0 / (m > n ? m - n : 1), M[CAL_MAX_PARAMS * CAL_MAX_PARAMS], du[CAL_MAX_PARAMS];
+        for (int a = 0; a < nf; a++) {
+            for (int b = 0; b < nf; b++)
+                M[a * nf + b] = A[fr[a] * n + fr[b]];
+            du[a] = -g[fr[a]];
+        }
+        if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', nf, 1, M, nf, du, 1) == 0) {
+            double q = 0;
+            for (int a = 0; a < nf; a++)
+                for (int b = 0; b < nf; b++)
+                    q += du[a] * A[fr[a] * n + fr[b]] * du[b];
+            if (q < 1e-2 * s2) {
+                memcpy(J_out, J, (size_t)m * n * sizeof *J);
+                *J_at_v = 1;
+                break;
+            }
+        }
         int taken = 0;
         for (int trial = 0; trial < 4 && !taken; trial++, lambda *= 10) {
-            double M[CAL_MAX_PARAMS * CAL_MAX_PARAMS], du[CAL_MAX_PARAMS], vals[CAL_MAX_PARAMS];
-            memcpy(M, A, sizeof(double) * n * n);
-            for (int a = 0; a < n; a++) {
-                M[a * n + a] += lambda * fmax(A[a * n + a], 1e-12);
-                du[a] = -g[a];
+            double vals[CAL_MAX_PARAMS];
+            for (int a = 0; a < nf; a++) {
+                for (int b = 0; b < nf; b++)
+                    M[a * nf + b] = A[fr[a] * n + fr[b]];
+                M[a * nf + a] += lambda * fmax(A[fr[a] * n + fr[a]], 1e-12);
+                du[a] = -g[fr[a]];
             }
-            if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', n, 1, M, n, du, 1) != 0)
+            if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', nf, 1, M, nf, du, 1) != 0)
                 continue;
-            for (int k = 0; k < n; k++)
-                vals[k] = cal_param_from_unit(&params[k], u0[k] + du[k]);
+            memcpy(vals, v, sizeof(double) * n);
+            for (int a = 0; a < nf; a++)
+                vals[fr[a]] = cal_param_from_unit(&params[fr[a]], u0[fr[a]] + du[a]);
             if ((rc = evaluate(e, vals, 0, NULL, &ev, err)))
                 goto done;
             if (ev.status == BS_OK && ev.ssr_fit < s0) {
@@ -772,7 +810,19 @@ int calibrate_fit(const CalProblem *p, CalParam *params, int n, CalResult *out, 
     int J_valid = 0;
     Objective o = {&e, params, n, err, 0, out->before.ssr_fit, {0}};
     memcpy(o.best_values, start, sizeof(double) * n);
-    if (n > 0) {
+    if (n > 0 && p->method == CAL_LEVENBERG_MARQUARDT) {
+        double ssr = out->before.ssr_fit;
+        J_polish = malloc(sizeof *J_polish * (size_t)e.n_fit * p->rec->n_channels * n);
+        if (!J_polish)
+            rc = bs_error(err, BS_ERR_RUN, "out of memory for the Jacobian");
+        if (rc || (rc = polish(&e, params, n, best, &ssr, LM_MAX_STEPS,
+                               p->max_evals > 0 ? p->max_evals : 200, J_polish, &J_valid, err))) {
+            free(J_polish);
+            evaluator_free(&e);
+            cal_result_free(out);
+            return rc;
+        }
+    } else if (n > 0) {
         nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)n);
         for (int k = 0; k < n; k++) {
             lo[k] = 0;
@@ -803,7 +853,7 @@ int calibrate_fit(const CalProblem *p, CalParam *params, int n, CalResult *out, 
             J_polish = malloc(sizeof *J_polish * (size_t)e.n_fit * p->rec->n_channels * n);
             if (!J_polish)
                 rc = bs_error(err, BS_ERR_RUN, "out of memory for the Jacobian");
-            if (rc || (rc = polish(&e, params, n, best, &ssr, p->polish_steps, J_polish, &J_valid, err))) {
+            if (rc || (rc = polish(&e, params, n, best, &ssr, p->polish_steps, INT_MAX, J_polish, &J_valid, err))) {
                 free(J_polish);
                 evaluator_free(&e);
                 cal_result_free(out);

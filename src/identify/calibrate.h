@@ -77,6 +77,8 @@ typedef struct CalParam {
     double sigma;                   /* standard uncertainty (INFINITY: not identifiable) */
 } CalParam;
 
+enum { CAL_BOBYQA = 0, CAL_LEVENBERG_MARQUARDT = 1 };
+
 typedef struct CalProblem {
     const char *scene_text;         /* the scene (JSON) */
     const char *source;             /* names it in messages */
@@ -95,6 +97,14 @@ typedef struct CalProblem {
     int polish_steps;               /* Levenberg-Marquardt steps after the optimiser (forward-
                                        difference Jacobian in the scaled values), each kept
                                        only when it lowers the SSR; 0: none */
+    int method;                     /* CAL_BOBYQA (0): the derivative-free optimiser, then
+                                       polish_steps; CAL_LEVENBERG_MARQUARDT: Levenberg-
+                                       Marquardt steps alone (forward-difference Jacobian, the
+                                       values on a bound held while the gradient pushes them
+                                       out) until the Gauss-Newton step is below 0.1 sigma or
+                                       no step lowers the SSR, within max_evals simulations:
+                                       fewer simulations on a smooth least-squares problem
+                                       started near its optimum (diagnose's fits) */
     const SimRest *warm;            /* the first equilibrium search starts here (NULL: from
                                        the scene's pose) */
     int fresh_searches;             /* 1: every search from the scene's pose (no rests: the

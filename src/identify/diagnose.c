@@ -109,6 +109,8 @@ static CalProblem problem_with(const CalSetup *s, const State *st, const Fixed *
     p.n_fixed = f->n;
     p.max_evals = opt->max_evals;
     p.initial_step = 0.1;
+    p.method = CAL_LEVENBERG_MARQUARDT; /* started near the optimum (the screen's step, the
+                                           round's state): a few Jacobians */
     return p;
 }
 
@@ -1594,6 +1596,9 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
             if (!a)
                 continue; /* the child failed */
             int sims = a->sims + (b ? b->sims : 0) + (c2 ? c2->sims : 0);
+            order[j]->start_sims[0] = a->sims;
+            order[j]->start_sims[1] = b ? b->sims : 0;
+            order[j]->start_sims[2] = c2 ? c2->sims : 0;
             if (a->rc == BS_OK && b && b->rc == BS_OK && b->bic < a->bic) {
                 kept[j] = b;
                 if (c2 && c2->rc == BS_OK && c2->bic < b->bic)
@@ -1637,6 +1642,7 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
                     if (!strcmp(o->params[k].path[0], dc->comp[c].path[0])) {
                         dc->comp[c].value = o->params[k].value;
                         dc->comp[c].sigma = o->params[k].sigma;
+                        dc->comp_refitted[c] = 1;
                     }
             const CalParam *q = &o->params[o->np - 1];
             dc->on_bound = diag_on_bound(q, dc->value);

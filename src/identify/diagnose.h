@@ -77,6 +77,8 @@ typedef struct DiagCandidate {
     double rms_err[RECORDING_MAX_CHANNELS];
     int n_comp;             /* the parameters it competes with at its site, fitted with it */
     CalParam comp[2];       /* (value and sigma filled by the fit) */
+    int comp_refitted[2];   /* 1: in the kept fit (value and sigma its); 0: the kept fit
+                               was the one without it (its value left as it was) */
     int on_bound;           /* the fitted value ended on a bound: -1 lower, 1 upper, 0 no */
     int have_start;         /* the fit starts from the level fit at its site: */
     double start_state[CAL_MAX_PARAMS]; /* the state's parameters there */
@@ -84,6 +86,8 @@ typedef struct DiagCandidate {
     double split_per_level; /* a damping term's value that takes half the damper's force at
                                its level 1 x its present one (0: not a damping term) */
     double base_ssr_fit, base_ssr_hold; /* the round's baseline (the state it was fitted on) */
+    int start_sims[3];      /* simulations of its fit from each start: alone, joint, split
+                               (0: that start not made) */
     int accepted;
     char verdict[512];      /* why it was or was not accepted */
 } DiagCandidate;

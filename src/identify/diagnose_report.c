@@ -203,8 +203,12 @@ char *diagnose_report_text(const CalSetup *s, const DiagnoseResult *r)
         if (d->fitted) {
             put(&b, "%-10s %s", "", d->verdict);
             for (int j = 0; j < d->n_comp; j++)
-                put(&b, "%s%s refitted with it: %.4g +- %.2g", j ? ", " : "; ", d->comp[j].name, d->comp[j].value,
-                    d->comp[j].sigma);
+                if (d->comp_refitted[j])
+                    put(&b, "; %s refitted with it: %.4g +- %.2g", d->comp[j].name, d->comp[j].value,
+                        d->comp[j].sigma);
+                else
+                    put(&b, "; %s kept as it was (the fit with it refitted had the higher BIC)",
+                        d->comp[j].name);
             if (refitted_later(r, d)) {
                 int j = found_index(r, d);
                 put(&b, "; refitted with the later rounds' findings: %.4g +- %.2g %s", r->found_value[j],
@@ -365,6 +369,10 @@ cJSON *diagnose_report_json(const CalSetup *s, const DiagnoseResult *r)
             num(o, "dbic", d->dbic);
             num(o, "ssr_held_out", d->ssr_hold);
             num(o, "held_out_change_percent", held_out_change(r, d));
+            cJSON *ss = cJSON_AddObjectToObject(o, "simulations_by_start");
+            cJSON_AddNumberToObject(ss, "alone", d->start_sims[0]);
+            cJSON_AddNumberToObject(ss, "joint", d->start_sims[1]);
+            cJSON_AddNumberToObject(ss, "split", d->start_sims[2]);
         }
         cJSON_AddBoolToObject(o, "found", d->accepted);
         if (refitted_later(r, d)) {
@@ -377,6 +385,8 @@ cJSON *diagnose_report_json(const CalSetup *s, const DiagnoseResult *r)
             cJSON_AddNumberToObject(o, "on_bound", d->on_bound);
             cJSON *cp = cJSON_AddArrayToObject(o, "refitted_with_it");
             for (int j = 0; j < d->n_comp; j++) {
+                if (!d->comp_refitted[j])
+                    continue;
                 cJSON *c = cJSON_CreateObject();
                 cJSON_AddStringToObject(c, "parameter", d->comp[j].name);
                 num(c, "value", d->comp[j].value);
