@@ -11,7 +11,7 @@
  *    damper's damping, the accelerometer's gain and delay) and three rounds: both
  *    effects are found within 15 % of the truth, and the --fit values come back
  *    at the truth's (mass 1 kg, gain 1, delay 0).
- * 2. With more --fit values than leave room for a candidate and two competitors
+ * 2. With more --fit values than leave room for a candidate and its DIAG_MAX_COMP competitors
  *    in one fit, diagnose refuses before any simulation, naming --fit and the
  *    limit. */
 #include "diagnose_testlib.h"
@@ -83,7 +83,7 @@ int main(void)
 
     /* more --fit values than a fit has room for: refused at once */
     CalParam many[CAL_MAX_PARAMS];
-    int n_many = CAL_MAX_PARAMS - 3; /* with the release amplitude: one too many */
+    int n_many = CAL_MAX_PARAMS - 1 - DIAG_MAX_COMP; /* with the release amplitude: one too many */
     for (int k = 0; k < n_many; k++)
         many[k] = fit[k % 4];
     opt.fit = many;
@@ -91,7 +91,7 @@ int main(void)
     BsError e2 = {0, ""};
     rc = diagnose_run(&s, &opt, &r, &e2);
     char limit[32];
-    snprintf(limit, sizeof limit, "at most %d", CAL_MAX_PARAMS - 4);
+    snprintf(limit, sizeof limit, "at most %d", CAL_MAX_PARAMS - 2 - DIAG_MAX_COMP);
     CHECK("too many --fit values: refused before any simulation, naming --fit and the limit",
           rc == BS_ERR_INPUT && r.sims == 0 && strstr(e2.message, "--fit") && strstr(e2.message, limit),
           "rc %d, %d simulations: %s", rc, r.sims, e2.message);

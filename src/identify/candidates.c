@@ -662,19 +662,16 @@ int candidate_competitors(const CandidateContext *ctx, const Candidate *c, CalPa
 {
     const CandidateKind *kind = &CANDIDATE_KINDS[c->kind];
     /* a spring's term (a cubic term, a dead zone) is fitted with its spring's stiffness
-       level. In the one-degree-of-freedom oscillator with a friction the model lacks too
-       (test_diagnose_two) round 1's pair takes up the friction's effect on the decay
-       (c3 1.12e6 for 8e5, level 0.982: with the decay wrong, how the frequency moves
-       with the amplitude is the fit's only lever), and round 2's joint refit of the
-       level, c3 and the friction must undo it: 24 evaluations a value stop at 0.029 N
-       for 0.02, 40 reach 0.0197 N and c3 8.23e5 (measured 2026-12-17). With the
-       damper's level beside them too, round 1 is right (c3 7.87e5, level 1.001, the
-       decay taken by the damper, 1.443), but round 2's friction then stops at 0.012-
-       0.014 N from both starts (the damper's 1.44 and half of it) whatever the budget
-       (24-40): the dampers' levels are not competitors of a spring's term yet. A dead
-       zone with its spring's level: the gap softens small motions, a stiffer spring all,
-       and the cubic term keeps the lower BIC where it is the truth (test_diagnose_cubic,
-       test_diagnose_two) */
+       level and the dampers' levels at its site: with a friction the model lacks too
+       (test_diagnose_two) how the frequency moves with the amplitude is the only lever a
+       pair of the spring's level and its term has on a wrong decay, and round 1 took up
+       part of the friction (c3 1.12e6 for 8e5); with the damper's level beside them the
+       damper takes the decay (c3 7.86e5) and round 2's Levenberg-Marquardt refit ends at
+       the friction (0.0204 N for 0.02, c3 8.03e5; BOBYQA stopped at 0.012-0.014 N along
+       the valley between the damper's level and the friction, measured 2026-12-17). A
+       dead zone with its spring's level: the gap softens small motions, a stiffer spring
+       all, and the cubic term keeps the lower BIC where it is the truth
+       (test_diagnose_cubic, test_diagnose_two) */
     if (c->level || kind->site != SITE_ELEMENT || max < 1)
         return 0;
     const Model *m = ctx->model;
@@ -692,7 +689,7 @@ int candidate_competitors(const CandidateContext *ctx, const Candidate *c, CalPa
             if ((pass == 0) != (j == c->site) || !same_site(m, c->site, j))
                 continue;
             const ForceElementDef *f = &m->force_elements[j];
-            if (f->law == adds || (spring ? j != c->site : !is_damping(f->law)))
+            if (f->law == adds || (spring ? j != c->site && !is_damping(f->law) : !is_damping(f->law)))
                 continue;
             int partner = c->partner >= 0 ? candidate_partner(m, j) : -1;
             Candidate lv;

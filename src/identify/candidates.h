@@ -102,7 +102,7 @@ void candidate_free(Candidate *c);
  * it: the levels (scales) of the elements attached as the element it sits beside or
  * changes, that one first — a damping term's: the dampers' and friction elements'
  * (not one of the law it adds); a spring's term's (a cubic term, a dead zone): its
- * spring's stiffness level (not yet the dampers' there: candidates.c says why). None
+ * spring's stiffness level, then the dampers' and friction elements' there. None
  * for a level itself, a beam or a sensor. Returns the count written to out (at most
  * max). */
 int candidate_competitors(const CandidateContext *ctx, const Candidate *c, CalParam *out, int max);

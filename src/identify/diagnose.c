@@ -440,7 +440,7 @@ static void screen_with(const ScreenBase *b, const double *col, const double *co
                         const int *comp_of, const double *comp_absent, DiagCandidate *dc,
                         const DiagnoseOptions *opt)
 {
-    for (int j = 0; j < 2; j++)
+    for (int j = 0; j < DIAG_MAX_COMP; j++)
         dc->screen_comp[j] = NAN;
     int m = b->m, k = 1 + n_comp + b->k;
     double *X = malloc(sizeof *X * (size_t)m * k);
@@ -565,7 +565,7 @@ typedef struct ScreenCtx {
 
 typedef struct ScreenOut {
     int screened, plausible, out_of_bounds, sims;
-    double gain, value, comp_value[2];
+    double gain, value, comp_value[DIAG_MAX_COMP];
 } ScreenOut;
 
 /* the level candidates' columns (phase 1): m doubles out */
@@ -622,9 +622,9 @@ static int screen_task(int i, void *vctx, void **out, size_t *len)
     }
     int sims = 0;
     if (!candidate_column(c->s, c->st, &dc, c->opt, c->base, col, &sims)) {
-        const double *comp[4];
-        int comp_of[4];
-        double comp_absent[4];
+        const double *comp[DIAG_MAX_COMP];
+        int comp_of[DIAG_MAX_COMP];
+        double comp_absent[DIAG_MAX_COMP];
         int n_comp = competitor_columns(c, c->n, &dc, comp, comp_of, comp_absent);
         screen_with(c->base, col, comp, n_comp, comp_of, comp_absent, &dc, c->opt);
     }
@@ -635,8 +635,8 @@ static int screen_task(int i, void *vctx, void **out, size_t *len)
     o->sims = sims;
     o->gain = dc.screen_gain;
     o->value = dc.screen_value;
-    o->comp_value[0] = dc.screen_comp[0];
-    o->comp_value[1] = dc.screen_comp[1];
+    for (int j = 0; j < DIAG_MAX_COMP; j++)
+        o->comp_value[j] = dc.screen_comp[j];
     *out = o;
     *len = sizeof *o;
     return 0;
@@ -1162,12 +1162,12 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
         st.n_params = 1;
     }
     /* the user's --fit values: fitted in the alignment and with every candidate; a
-       candidate's fit adds itself and up to two competitors */
-    if (st.n_params + opt.n_fit + 3 > CAL_MAX_PARAMS) {
+       candidate's fit adds itself and up to DIAG_MAX_COMP competitors */
+    if (st.n_params + opt.n_fit + 1 + DIAG_MAX_COMP > CAL_MAX_PARAMS) {
         rc = bs_error(err, BS_ERR_INPUT, "--fit: %d values%s leave no room for a candidate and its "
                       "competitors in one fit of at most %d values (at most %d --fit values)", opt.n_fit,
                       st.n_params ? " with the release amplitude" : "", CAL_MAX_PARAMS,
-                      CAL_MAX_PARAMS - 3 - st.n_params);
+                      CAL_MAX_PARAMS - 1 - DIAG_MAX_COMP - st.n_params);
         goto done;
     }
     for (int k = 0; k < opt.n_fit; k++) {
@@ -1319,7 +1319,7 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
     if ((rc = element_stats(s, &st, stats, n_elems, &res->sims, err)))
         goto done;
     for (int round = 1; round <= opt.max_rounds && res->n_found < DIAG_MAX_FOUND; round++) {
-        if (st.n_params + 3 > CAL_MAX_PARAMS) {
+        if (st.n_params + 1 + DIAG_MAX_COMP > CAL_MAX_PARAMS) {
             add_line(res, "round %d not made: the state holds %d fitted values (release amplitude, --fit "
                      "values, the effects found and their levels), and a candidate's fit with its "
                      "competitors would pass the %d values a fit takes", round, st.n_params,
@@ -1363,7 +1363,7 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
             dc->cand = scratch[i];
             dc->round = round;
             dc->signature = CANDIDATE_KINDS[dc->cand.kind].test(&res->signature);
-            dc->n_comp = candidate_competitors(&ctx, &dc->cand, dc->comp, 2);
+            dc->n_comp = candidate_competitors(&ctx, &dc->cand, dc->comp, DIAG_MAX_COMP);
             /* half the damper's work moved into the new term: a friction force F
                dissipates 4 F A a cycle against the damper's pi c w A^2, a quadratic c2
                (8/3) c2 w^2 A^3; with A w ~ sqrt 2 v_rms and c v_rms ~ T_rms */
@@ -1440,8 +1440,8 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
                 dc->screen_value = o->value;
                 dc->plausible = o->plausible;
                 dc->screen_value_out = o->out_of_bounds;
-                dc->screen_comp[0] = o->comp_value[0];
-                dc->screen_comp[1] = o->comp_value[1];
+                for (int k = 0; k < DIAG_MAX_COMP; k++)
+                    dc->screen_comp[k] = o->comp_value[k];
                 res->sims_screen += o->sims;
             }
             free(outs[j]);
@@ -1533,7 +1533,8 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
                         for (int k = 0; k < st.n_params; k++)
                             dc->start_state[k] = o->params[k].value;
                         dc->comp_start[0] = o->value;
-                        dc->comp_start[1] = dc->n_comp > 1 ? dc->comp[1].start : 0;
+                        for (int k = 1; k < DIAG_MAX_COMP; k++)
+                            dc->comp_start[k] = k < dc->n_comp ? dc->comp[k].start : 0;
                     }
                     if (joint[j] < 0) {
                         joint[j] = n_job;

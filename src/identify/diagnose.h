@@ -60,6 +60,10 @@ typedef struct DiagnoseOptions {
 
 DiagnoseOptions diagnose_options_default(void);
 
+#define DIAG_MAX_COMP 3     /* competitors of a candidate fitted with it: the levels of the
+                               other elements at its site (the rubber mounts: spring,
+                               damping, friction) */
+
 typedef struct DiagCandidate {
     Candidate cand;
     int round;              /* 1, 2, ... */
@@ -67,7 +71,7 @@ typedef struct DiagCandidate {
     int screened;           /* simulated for the screen */
     double screen_gain;     /* predicted fraction of the SSR removed */
     double screen_value;    /* the Gauss-Newton step's value */
-    double screen_comp[2];  /* its competitors' values in the same step (NAN: none) */
+    double screen_comp[DIAG_MAX_COMP];  /* its competitors' values in the same step (NAN: none) */
     int plausible;
     int screen_value_out;   /* the step's value is outside the bounds (a negative friction) */
     int fitted;
@@ -76,13 +80,13 @@ typedef struct DiagCandidate {
     double bic, dbic;       /* dbic: against the round's baseline */
     double rms_err[RECORDING_MAX_CHANNELS];
     int n_comp;             /* the parameters it competes with at its site, fitted with it */
-    CalParam comp[2];       /* (value and sigma filled by the fit) */
-    int comp_refitted[2];   /* 1: in the kept fit (value and sigma its); 0: the kept fit
+    CalParam comp[DIAG_MAX_COMP];       /* (value and sigma filled by the fit) */
+    int comp_refitted[DIAG_MAX_COMP];   /* 1: in the kept fit (value and sigma its); 0: the kept fit
                                was the one without it (its value left as it was) */
     int on_bound;           /* the fitted value ended on a bound: -1 lower, 1 upper, 0 no */
     int have_start;         /* the fit starts from the level fit at its site: */
     double start_state[CAL_MAX_PARAMS]; /* the state's parameters there */
-    double comp_start[2];   /* and its competitors' */
+    double comp_start[DIAG_MAX_COMP];   /* and its competitors' */
     double split_per_level; /* a damping term's value that takes half the damper's force at
                                its level 1 x its present one (0: not a damping term) */
     double base_ssr_fit, base_ssr_hold; /* the round's baseline (the state it was fitted on) */
