@@ -187,10 +187,19 @@ static const CommandHelp HELP[] = {
      "One self-contained HTML page (DIR/report.html) of a run, sweep or comparison folder.\n",
      REPORT_OPTS},
     {"diagnose",
-     "usage: boomsim diagnose [SCENE] REC.csv [--sensor NAME ...] [--drive INPUT=COLUMN ...]\n"
-     "         [-o DIR] [--set ...]\n"
+     "usage: boomsim diagnose [SCENE] REC.csv [--fit PATH[=LO:HI] ...] [--sensor NAME ...]\n"
+     "         [--drive INPUT=COLUMN ...] [--from S] [--to S] [--max-shift S] [--max-evals N]\n"
+     "         [--max-fits N] [--rounds N] [--only KIND,KIND] [--holdout N] [--jobs N]\n"
+     "         [--set PATH=VALUE ...] [-o DIR] [--no-plots] [--quiet]\n"
      "Locates where a recording and the scene differ, names the missing physics and fits\n"
-     "it (docs/diagnose.md).\n",
+     "it: DIR/report.txt, report.json, calibrated.json and plots (docs/diagnose.md).\n"
+     "  --fit PATH[=LO:HI]  a value fitted in the alignment and with every candidate\n"
+     "  --max-evals N       simulations per candidate fit (default 60)\n"
+     "  --max-fits N        candidates fitted a round, besides their sites' levels (default 2)\n"
+     "  --rounds N          rounds, each looking for one more effect (default 2)\n"
+     "  --only KIND,KIND    candidate kinds by name\n"
+     "  --holdout N         the window in 4N blocks, every 4th held out of the fits (default 3)\n"
+     "  --jobs N            fits at a time (default: the processors)\n",
      DIAGNOSE_OPTS},
 };
 enum { N_HELP = sizeof HELP / sizeof HELP[0] };

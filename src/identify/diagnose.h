@@ -41,7 +41,7 @@
 #include "identify/candidates.h"
 
 typedef struct DiagnoseOptions {
-    int max_evals;          /* simulations per candidate fit, default 30 */
+    int max_evals;          /* simulations per candidate fit, default 60 */
     int max_fits;           /* candidates fitted per round, default 3 */
     int max_rounds;         /* effects found one after the other, default 2 */
     double min_screen;      /* default 0.02 */
