@@ -2,7 +2,10 @@
  * a damper and the release amplitude recovered from a synthetic release test
  * (with its shift and offset), a sensor gain whose Gauss-Newton uncertainty
  * has a closed form, a test driven by a recorded force, and the command's
- * calibrated.json reproducing the fit. */
+ * calibrated.json reproducing the fit. The damper's fit again by Levenberg-Marquardt
+ * steps (diagnose's method), its Jacobians' columns in one process and in two: the
+ * same truth recovered, in fewer simulations than BOBYQA's, and the two the same
+ * (a child's column is the same simulation). */
 #include "identify/calibrate.h"
 #include "check.h"
 #include "identify/synth.h"
@@ -92,7 +95,41 @@ int main(void)
               r.before.rms_err[0]);
         CHECK("BIC falls", r.bic < r.bic_before, "%.6g -> %.6g", r.bic_before, r.bic);
     }
+    int bobyqa_sims = r.n_evals;
     cal_result_free(&r);
+    double lm_value[2][2] = {{0}}, lm_sigma[2] = {0};
+    for (int jobs = 1; jobs <= 2; jobs++) {
+        CalProblem q = s.problem;
+        q.method = CAL_LEVENBERG_MARQUARDT;
+        q.jobs = jobs;
+        p[0].start = 0.5;
+        p[1].start = 1;
+        rc = calibrate_fit(&q, p, 2, &r, &err);
+        char name[160];
+        snprintf(name, sizeof name, "Levenberg-Marquardt, %d process%s: the fit runs", jobs, jobs > 1 ? "es" : "");
+        CHECK(name, rc == BS_OK, "%s", err.message);
+        if (rc == BS_OK) {
+            snprintf(name, sizeof name, "Levenberg-Marquardt, %d process%s: damping recovered (truth 0.8)", jobs,
+                     jobs > 1 ? "es" : "");
+            CHECK_REL(name, p[0].value, 0.8, 0.01);
+            snprintf(name, sizeof name, "Levenberg-Marquardt, %d process%s: release scale recovered (truth 1.07)",
+                     jobs, jobs > 1 ? "es" : "");
+            CHECK_REL(name, p[1].value, 1.07, 0.005);
+            snprintf(name, sizeof name, "Levenberg-Marquardt, %d process%s: fewer simulations than BOBYQA's %d",
+                     jobs, jobs > 1 ? "es" : "", bobyqa_sims);
+            CHECK(name, r.n_evals < bobyqa_sims, "%d", r.n_evals);
+            lm_value[jobs - 1][0] = p[0].value;
+            lm_value[jobs - 1][1] = p[1].value;
+            lm_sigma[jobs - 1] = p[0].sigma;
+        }
+        cal_result_free(&r);
+    }
+    CHECK_REL("Levenberg-Marquardt: the damping the same in two processes as in one", lm_value[1][0],
+              lm_value[0][0], 1e-6);
+    CHECK_REL("Levenberg-Marquardt: the release scale the same in two processes as in one", lm_value[1][1],
+              lm_value[0][1], 1e-6);
+    CHECK_REL("Levenberg-Marquardt: the damping's sigma the same in two processes as in one", lm_sigma[1],
+              lm_sigma[0], 1e-3);
 
     /* 2. a sensor gain: linear in the gain, so Gauss-Newton's sigma is exact:
        sigma_g = sigma_noise / sqrt(sum (z - mean z)^2) with z the noiseless signal */

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "base/fileio.h"
+#include "base/parallel.h"
 #include "engine/run.h"
 #include "scene/scene_edit.h"
 
@@ -656,6 +657,84 @@ done:
 }
 
 
+/* One column of the Jacobian at v (child side of parallel_run): the residuals with
+   value k stepped by h[k] in the scaled values, then the simulations it made. */
+typedef struct ColumnCtx {
+    Evaluator *e;
+    const CalParam *params;
+    int n, m;
+    const double *v, *u0, *h;
+} ColumnCtx;
+
+static int column_task(int k, void *vctx, void **out, size_t *len)
+{
+    ColumnCtx *c = vctx;
+    double *rp = malloc(sizeof *rp * ((size_t)c->m + 1)), vals[CAL_MAX_PARAMS];
+    if (!rp)
+        return 1;
+    memcpy(vals, c->v, sizeof(double) * c->n);
+    vals[k] = cal_param_from_unit(&c->params[k], c->u0[k] + c->h[k]);
+    CalEval ev;
+    memset(&ev, 0, sizeof ev);
+    BsError err = {0, ""};
+    int sims0 = c->e->sims;
+    if (evaluate(c->e, vals, 0, rp, &ev, &err)) {
+        free(rp);
+        return 1;
+    }
+    rp[c->m] = c->e->sims - sims0;
+    *out = rp;
+    *len = sizeof *rp * ((size_t)c->m + 1);
+    return 0;
+}
+
+/* The Jacobian dr/du at v by forward differences (r0: the residuals at v, the last
+   run), its columns in up to e->p->jobs processes; u0 filled. */
+static int jacobian(Evaluator *e, const CalParam *params, int n, const double *v, const double *r0,
+                    double *u0, double *J, double *rp, BsError *err)
+{
+    int m = e->n_fit * e->p->rec->n_channels;
+    double h[CAL_MAX_PARAMS];
+    for (int k = 0; k < n; k++) {
+        u0[k] = cal_param_to_unit(&params[k], v[k]);
+        h[k] = u0[k] + 1e-3 <= 1 ? 1e-3 : -1e-3;
+    }
+    void *outs[CAL_MAX_PARAMS] = {0};
+    size_t lens[CAL_MAX_PARAMS] = {0};
+    int done[CAL_MAX_PARAMS] = {0};
+    if (e->p->jobs > 1 && n > 1) {
+        ColumnCtx ctx = {e, params, n, m, v, u0, h};
+        BsError perr = {0, ""}; /* a failed child's column is made here */
+        if (parallel_run(n, e->p->jobs, column_task, &ctx, outs, lens, &perr) == BS_OK)
+            for (int k = 0; k < n; k++) {
+                if (!outs[k] || lens[k] != sizeof(double) * ((size_t)m + 1))
+                    continue;
+                const double *col = outs[k];
+                for (int i = 0; i < m; i++)
+                    J[(size_t)i * n + k] = (col[i] - r0[i]) / h[k];
+                e->sims += (int)col[m];
+                done[k] = 1;
+            }
+        for (int k = 0; k < n; k++)
+            free(outs[k]);
+    }
+    for (int k = 0; k < n; k++) { /* here: one process, or a child that failed */
+        if (done[k])
+            continue;
+        double vals[CAL_MAX_PARAMS];
+        memcpy(vals, v, sizeof(double) * n);
+        vals[k] = cal_param_from_unit(&params[k], u0[k] + h[k]);
+        CalEval ev;
+        memset(&ev, 0, sizeof ev);
+        int rc = evaluate(e, vals, 0, rp, &ev, err);
+        if (rc)
+            return rc;
+        for (int i = 0; i < m; i++)
+            J[(size_t)i * n + k] = (rp[i] - r0[i]) / h[k];
+    }
+    return BS_OK;
+}
+
 /* Levenberg-Marquardt steps from v (CalProblem.polish_steps and method); v and *ssr
    updated in place. Down a long valley a derivative-free optimiser stops short; a
    step along the Jacobian goes down it. At most max_steps steps and max_sims
@@ -685,16 +764,8 @@ static int polish(Evaluator *e, const CalParam *params, int n, double *v, double
         if (ev.status != BS_OK || e->sims - sims0 + n + 1 > max_sims)
             break;
         double s0 = ev.ssr_fit, u0[CAL_MAX_PARAMS];
-        for (int k = 0; k < n; k++) {
-            u0[k] = cal_param_to_unit(&params[k], v[k]);
-            double h = u0[k] + 1e-3 <= 1 ? 1e-3 : -1e-3, vals[CAL_MAX_PARAMS];
-            memcpy(vals, v, sizeof(double) * n);
-            vals[k] = cal_param_from_unit(&params[k], u0[k] + h);
-            if ((rc = evaluate(e, vals, 0, rp, &ev, err)))
-                goto done;
-            for (int i = 0; i < m; i++)
-                J[(size_t)i * n + k] = (rp[i] - r0[i]) / h;
-        }
+        if ((rc = jacobian(e, params, n, v, r0, u0, J, rp, err)))
+            goto done;
         double A[CAL_MAX_PARAMS * CAL_MAX_PARAMS], g[CAL_MAX_PARAMS];
         for (int a = 0; a < n; a++) {
             g[a] = 0;

@@ -105,6 +105,8 @@ typedef struct CalProblem {
                                        no step lowers the SSR, within max_evals simulations:
                                        fewer simulations on a smooth least-squares problem
                                        started near its optimum (diagnose's fits) */
+    int jobs;                       /* processes a Levenberg-Marquardt Jacobian's columns run
+                                       in (parallel_run; 0 or 1: one after the other here) */
     const SimRest *warm;            /* the first equilibrium search starts here (NULL: from
                                        the scene's pose) */
     int fresh_searches;             /* 1: every search from the scene's pose (no rests: the

@@ -511,12 +511,13 @@ static int fit_size(const State *st, const DiagCandidate *dc)
 
 /* Fits a candidate with the state's parameters and its competitors (child side). */
 static int fit_candidate(const CalSetup *s, const State *st, const DiagCandidate *dc,
-                         const DiagnoseOptions *opt, CalParam *params_out, int *n_out, CalResult *res,
-                         BsError *err)
+                         const DiagnoseOptions *opt, int jobs, CalParam *params_out, int *n_out,
+                         CalResult *res, BsError *err)
 {
     Fixed f;
     fixed_make(s, st, &dc->cand, &f);
     CalProblem p = problem_with(s, st, &f, opt);
+    p.jobs = jobs;
     if (fit_size(st, dc) > CAL_MAX_PARAMS)
         return bs_error(err, BS_ERR_INPUT, "%s %s: its fit would hold %d values, more than %d",
                         CANDIDATE_KINDS[dc->cand.kind].name, dc->cand.where, fit_size(st, dc),
@@ -659,6 +660,7 @@ typedef struct FitCtx {
     const State *st;
     const FitJob *job;
     const DiagnoseOptions *opt;
+    int jobs_per_fit;             /* processes each fit's Jacobians may use */
 } FitCtx;
 
 /* a fit's result, the prediction (rec.n x channels doubles) after it */
@@ -680,7 +682,7 @@ static int fit_task(int i, void *vctx, void **out, size_t *len)
     CalResult r;
     memset(&r, 0, sizeof r);
     BsError e = {0, ""};
-    o->rc = fit_candidate(c->s, c->st, &c->job[i].d, c->opt, o->params, &o->np, &r, &e);
+    o->rc = fit_candidate(c->s, c->st, &c->job[i].d, c->opt, c->jobs_per_fit, o->params, &o->np, &r, &e);
     o->sims = r.n_evals;
     snprintf(o->message, sizeof o->message, "%.1000s", e.message);
     if (o->rc == BS_OK) {
@@ -1177,6 +1179,7 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
     Fixed f;
     fixed_make(s, &st, NULL, &f);
     CalProblem p = problem_with(s, &st, &f, &opt);
+    p.jobs = opt.jobs; /* the alignment runs alone: its Jacobians' columns side by side */
     /* the window and the recording's dominant frequency */
     int w0, w1;
     calibrate_setup_window(s, &w0, &w1);
@@ -1571,7 +1574,8 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
                     }
                 for (int i = 0; i < n_now; i++)
                     sorted[i] = job[by_size[i]];
-                FitCtx fc = {s, &st, sorted, &opt};
+                /* fewer fits than processes: the rest run their Jacobians' columns */
+                FitCtx fc = {s, &st, sorted, &opt, n_now > 0 && n_now < opt.jobs ? opt.jobs / n_now : 1};
                 rc = parallel_run(n_now, opt.jobs, fit_task, &fc, souts, slens, err);
                 for (int i = 0; i < n_now; i++) {
                     outs[by_size[i]] = souts[i];
