@@ -600,63 +600,6 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
     return ev.ssr_fit;
 }
 
-/* Gauss-Newton covariance of the values at v: J = dr/du given (the polish's, made
-   at v), or by forward differences in u from the residual at v (the point just
-   simulated: no run of its own), a step of 1e-3 inwards from a bound. */
-static int covariance(Evaluator *e, const CalParam *params, int n, const double *v,
-                      double s2, const double *J_at_v, double *cov, BsError *err)
-{
-    int m = e->n_fit * e->p->rec->n_channels;
-    double *J = malloc((size_t)m * n * sizeof *J);
-    double *rp = malloc((size_t)m * sizeof *rp), *r0 = malloc((size_t)m * sizeof *r0);
-    int rc = BS_OK;
-    if (!J || !rp || !r0) {
-        rc = bs_error(err, BS_ERR_RUN, "out of memory for the Jacobian");
-        goto done;
-    }
-    if (J_at_v) {
-        memcpy(J, J_at_v, (size_t)m * n * sizeof *J);
-    } else {
-        CalEval ev;
-        memset(&ev, 0, sizeof ev);
-        if ((rc = evaluate(e, v, 0, r0, &ev, err)))
-            goto done;
-        for (int k = 0; k < n; k++) {
-            double u0 = cal_param_to_unit(&params[k], v[k]);
-            double h = u0 + 1e-3 <= 1 ? 1e-3 : -1e-3, vals[CAL_MAX_PARAMS];
-            memcpy(vals, v, sizeof(double) * n);
-            vals[k] = cal_param_from_unit(&params[k], u0 + h);
-            if ((rc = evaluate(e, vals, 0, rp, &ev, err)))
-                goto done;
-            for (int i = 0; i < m; i++)
-                J[(size_t)i * n + k] = (rp[i] - r0[i]) / h;
-        }
-    }
-    /* A = J^T J (u units), inverted by Cholesky */
-    double A[CAL_MAX_PARAMS * CAL_MAX_PARAMS];
-    for (int a = 0; a < n; a++)
-        for (int b = 0; b <= a; b++) {
-            double s = 0;
-            for (int i = 0; i < m; i++)
-                s += J[(size_t)i * n + a] * J[(size_t)i * n + b];
-            A[a * n + b] = A[b * n + a] = s;
-        }
-    int ok = LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'L', n, A, n) == 0 &&
-             LAPACKE_dpotri(LAPACK_ROW_MAJOR, 'L', n, A, n) == 0;
-    for (int a = 0; a < n; a++)
-        for (int b = 0; b < n; b++) {
-            double inv = a >= b ? A[a * n + b] : A[b * n + a];
-            cov[a * n + b] = ok ? s2 * inv * cal_param_unit_slope(&params[a], v[a]) * cal_param_unit_slope(&params[b], v[b])
-                                : (a == b ? INFINITY : 0);
-        }
-done:
-    free(J);
-    free(rp);
-    free(r0);
-    return rc;
-}
-
-
 /* One column of the Jacobian at v (child side of parallel_run): the residuals with
    value k stepped by h[k] in the scaled values, then the simulations it made. */
 typedef struct ColumnCtx {
@@ -734,6 +677,54 @@ static int jacobian(Evaluator *e, const CalParam *params, int n, const double *v
     }
     return BS_OK;
 }
+
+/* Gauss-Newton covariance of the values at v: J = dr/du given (the polish's, made
+   at v), or by forward differences in u from the residual at v (the point just
+   simulated: no run of its own), a step of 1e-3 inwards from a bound. */
+static int covariance(Evaluator *e, const CalParam *params, int n, const double *v,
+                      double s2, const double *J_at_v, double *cov, BsError *err)
+{
+    int m = e->n_fit * e->p->rec->n_channels;
+    double *J = malloc((size_t)m * n * sizeof *J);
+    double *rp = malloc((size_t)m * sizeof *rp), *r0 = malloc((size_t)m * sizeof *r0);
+    int rc = BS_OK;
+    if (!J || !rp || !r0) {
+        rc = bs_error(err, BS_ERR_RUN, "out of memory for the Jacobian");
+        goto done;
+    }
+    if (J_at_v) {
+        memcpy(J, J_at_v, (size_t)m * n * sizeof *J);
+    } else {
+        CalEval ev;
+        memset(&ev, 0, sizeof ev);
+        double u0[CAL_MAX_PARAMS];
+        if ((rc = evaluate(e, v, 0, r0, &ev, err)) || (rc = jacobian(e, params, n, v, r0, u0, J, rp, err)))
+            goto done;
+    }
+    /* A = J^T J (u units), inverted by Cholesky */
+    double A[CAL_MAX_PARAMS * CAL_MAX_PARAMS];
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b <= a; b++) {
+            double s = 0;
+            for (int i = 0; i < m; i++)
+                s += J[(size_t)i * n + a] * J[(size_t)i * n + b];
+            A[a * n + b] = A[b * n + a] = s;
+        }
+    int ok = LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'L', n, A, n) == 0 &&
+             LAPACKE_dpotri(LAPACK_ROW_MAJOR, 'L', n, A, n) == 0;
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++) {
+            double inv = a >= b ? A[a * n + b] : A[b * n + a];
+            cov[a * n + b] = ok ? s2 * inv * cal_param_unit_slope(&params[a], v[a]) * cal_param_unit_slope(&params[b], v[b])
+                                : (a == b ? INFINITY : 0);
+        }
+done:
+    free(J);
+    free(rp);
+    free(r0);
+    return rc;
+}
+
 
 /* Levenberg-Marquardt steps from v (CalProblem.polish_steps and method); v and *ssr
    updated in place. Down a long valley a derivative-free optimiser stops short; a
