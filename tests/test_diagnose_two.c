@@ -1,7 +1,8 @@
 /* test_diagnose_two.c — two effects the scene lacks at once, Coulomb friction
  * at the damper and a hardening cubic spring, in the one-degree-of-freedom
  * release test with noise: diagnose must find both (one round each), each
- * within 15 % of the truth, and cut the RMS error at least threefold. The report's
+ * within 15 % of the truth, cut the RMS error at least threefold and leave the
+ * noise (0.05 mm, within 10 %: the joint refit of round 2 converges). The report's
  * table shows round 1's candidates, then round 2's, and the first effect with its
  * round-1 value and the value the second round refitted it to (both files). */
 #include <math.h>
@@ -38,7 +39,7 @@ int main(void)
     double before = r.baseline.rms_err[0], after = r.final.rms_err[0];
     CHECK("the RMS error falls at least threefold", before >= 3 * after, "%.4g m -> %.4g m (%.1f x)", before,
           after, before / after);
-    CHECK_REL("after: the error near the noise (0.05 mm; the joint refit stops at its budget)", after, 5e-5, 0.5);
+    CHECK_REL("after: the error at the noise (0.05 mm) within 10 %: the joint refit converged", after, 5e-5, 0.1);
     /* the table, round by round: round 1's rows before round 2's, and the first effect
        with its round-1 value and the value the second round refitted it to */
     char *text = diagnose_report_text(&s, &r);
