@@ -44,7 +44,8 @@ test: deps
 	@$(MAKE) --no-print-directory $(TESTS) $(PROGRAMS)
 	@tests/run.sh tests/check_layers.sh $(TESTS) tests/test_slurm.sh
 
-bench: deps
+bench:
+	@scripts/install-deps.sh bench
 	@$(MAKE) --no-print-directory $(PROGRAMS)
 	@bench/run.sh $(BUILD)/boomsim
 

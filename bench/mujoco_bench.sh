@@ -2,8 +2,8 @@
 # The default scene's boom (2 x 20 segments, both bending axes) as a MuJoCo
 # model, timed over as many steps as the whole track, against boomsim's full
 # default scene at 20 segments (issue 3, Speed). Figures only; nothing here
-# passes or fails. Needs Debian's libmujoco-dev (optional, not installed by
-# scripts/install-deps.sh); without it, one line says it was skipped.
+# passes or fails. Needs Debian's libmujoco-dev (make bench installs it:
+# scripts/install-deps.sh bench); without it, one line says it was skipped.
 #   bench/mujoco_bench.sh [BOOMSIM]      (bench/run.sh passes build/boomsim)
 set -u
 boomsim=${1:-build/boomsim}
