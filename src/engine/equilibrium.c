@@ -200,15 +200,13 @@ void equilibrium_restore(Sim *sim, const SimRest *r)
     const double *x = r->x;
     for (int i = 0; i < m->n_bodies; i++)
         x = pose_restore(sim->body[i], x);
-    const double *proxy_x[64]; /* each beam's proxies' values, restored last */
+    const double *beams_x = x; /* the booms' values: the proxies' are restored last */
     for (int k = 0; k < m->n_beams; k++) {
         BoomState *b = &sim->boom[k];
         for (int i = 0; i < b->n; i++)
             b->q[i] = *x++;
         for (int i = 0; i < 2 * b->ode_joints; i++)
             x = pose_restore(b->seg[i], x);
-        if (k < 64)
-            proxy_x[k] = x;
         x += 7 * ((b->proxy_x != 0) + (b->proxy_xz != 0));
     }
     for (int i = 0; i < m->n_tires; i++) {
@@ -220,12 +218,13 @@ void equilibrium_restore(Sim *sim, const SimRest *r)
     zero_velocities(sim);
     /* the proxies where the search that found r left them (zero_velocities put them
        back on their carriers) */
-    for (int k = 0; k < m->n_beams && k < 64; k++) {
+    x = beams_x;
+    for (int k = 0; k < m->n_beams; k++) {
         BoomState *b = &sim->boom[k];
-        const double *px = proxy_x[k];
+        x += b->n + 7 * 2 * b->ode_joints;
         dBodyID proxies[2] = {b->proxy_x, b->proxy_xz};
         for (int i = 0; i < 2; i++)
             if (proxies[i])
-                px = pose_restore(proxies[i], px);
+                x = pose_restore(proxies[i], x);
     }
 }

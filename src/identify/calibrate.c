@@ -600,6 +600,18 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
     return ev.ssr_fit;
 }
 
+/* The residuals rp with value k of v moved to u in the scaled values. */
+static int stepped_residuals(Evaluator *e, const CalParam *params, int n, const double *v, int k, double u,
+                             double *rp, BsError *err)
+{
+    double vals[CAL_MAX_PARAMS];
+    memcpy(vals, v, sizeof(double) * n);
+    vals[k] = cal_param_from_unit(&params[k], u);
+    CalEval ev;
+    memset(&ev, 0, sizeof ev);
+    return evaluate(e, vals, 0, rp, &ev, err);
+}
+
 /* One column of the Jacobian at v (child side of parallel_run): the residuals with
    value k stepped by h[k] in the scaled values, then the simulations it made. */
 typedef struct ColumnCtx {
@@ -612,16 +624,12 @@ typedef struct ColumnCtx {
 static int column_task(int k, void *vctx, void **out, size_t *len)
 {
     ColumnCtx *c = vctx;
-    double *rp = malloc(sizeof *rp * ((size_t)c->m + 1)), vals[CAL_MAX_PARAMS];
+    double *rp = malloc(sizeof *rp * ((size_t)c->m + 1));
     if (!rp)
         return 1;
-    memcpy(vals, c->v, sizeof(double) * c->n);
-    vals[k] = cal_param_from_unit(&c->params[k], c->u0[k] + c->h[k]);
-    CalEval ev;
-    memset(&ev, 0, sizeof ev);
     BsError err = {0, ""};
     int sims0 = c->e->sims;
-    if (evaluate(c->e, vals, 0, rp, &ev, &err)) {
+    if (stepped_residuals(c->e, c->params, c->n, c->v, k, c->u0[k] + c->h[k], rp, &err)) {
         free(rp);
         return 1;
     }
@@ -664,12 +672,7 @@ static int jacobian(Evaluator *e, const CalParam *params, int n, const double *v
     for (int k = 0; k < n; k++) { /* here: one process, or a child that failed */
         if (done[k])
             continue;
-        double vals[CAL_MAX_PARAMS];
-        memcpy(vals, v, sizeof(double) * n);
-        vals[k] = cal_param_from_unit(&params[k], u0[k] + h[k]);
-        CalEval ev;
-        memset(&ev, 0, sizeof ev);
-        int rc = evaluate(e, vals, 0, rp, &ev, err);
+        int rc = stepped_residuals(e, params, n, v, k, u0[k] + h[k], rp, err);
         if (rc)
             return rc;
         for (int i = 0; i < m; i++)
@@ -726,6 +729,22 @@ done:
 }
 
 
+/* The Levenberg-Marquardt step du of the free values fr (nf of n) from A = J'J and
+   g = J'r: (A_ff + lambda diag A_ff) du = -g_f; lambda 0: the Gauss-Newton step.
+   0 when solved. */
+static int lm_step(const double *A, const double *g, int n, const int *fr, int nf, double lambda,
+                   double *du)
+{
+    double M[CAL_MAX_PARAMS * CAL_MAX_PARAMS];
+    for (int a = 0; a < nf; a++) {
+        for (int b = 0; b < nf; b++)
+            M[a * nf + b] = A[fr[a] * n + fr[b]];
+        M[a * nf + a] += lambda * fmax(A[fr[a] * n + fr[a]], 1e-12);
+        du[a] = -g[fr[a]];
+    }
+    return LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', nf, 1, M, nf, du, 1) != 0;
+}
+
 /* Levenberg-Marquardt steps from v (CalProblem.polish_steps and method); v and *ssr
    updated in place. Down a long valley a derivative-free optimiser stops short; a
    step along the Jacobian goes down it. At most max_steps steps and max_sims
@@ -780,13 +799,8 @@ static int polish(Evaluator *e, const CalParam *params, int n, double *v, double
             break;
         }
         /* the Gauss-Newton step's size in sigma: converged below 0.1 */
-        double s2 = s0 / (m > n ? m - n : 1), M[CAL_MAX_PARAMS * CAL_MAX_PARAMS], du[CAL_MAX_PARAMS];
-        for (int a = 0; a < nf; a++) {
-            for (int b = 0; b < nf; b++)
-                M[a * nf + b] = A[fr[a] * n + fr[b]];
-            du[a] = -g[fr[a]];
-        }
-        if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', nf, 1, M, nf, du, 1) == 0) {
+        double s2 = s0 / (m > n ? m - n : 1), du[CAL_MAX_PARAMS];
+        if (lm_step(A, g, n, fr, nf, 0, du) == 0) {
             double q = 0;
             for (int a = 0; a < nf; a++)
                 for (int b = 0; b < nf; b++)
@@ -800,13 +814,7 @@ static int polish(Evaluator *e, const CalParam *params, int n, double *v, double
         int taken = 0;
         for (int trial = 0; trial < 4 && !taken; trial++, lambda *= 10) {
             double vals[CAL_MAX_PARAMS];
-            for (int a = 0; a < nf; a++) {
-                for (int b = 0; b < nf; b++)
-                    M[a * nf + b] = A[fr[a] * n + fr[b]];
-                M[a * nf + a] += lambda * fmax(A[fr[a] * n + fr[a]], 1e-12);
-                du[a] = -g[fr[a]];
-            }
-            if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', nf, 1, M, nf, du, 1) != 0)
+            if (lm_step(A, g, n, fr, nf, lambda, du))
                 continue;
             memcpy(vals, v, sizeof(double) * n);
             for (int a = 0; a < nf; a++)
@@ -872,19 +880,8 @@ int calibrate_fit(const CalProblem *p, CalParam *params, int n, CalResult *out, 
     int J_valid = 0;
     Objective o = {&e, params, n, err, 0, out->before.ssr_fit, {0}};
     memcpy(o.best_values, start, sizeof(double) * n);
-    if (n > 0 && p->method == CAL_LEVENBERG_MARQUARDT) {
-        double ssr = out->before.ssr_fit;
-        J_polish = malloc(sizeof *J_polish * (size_t)e.n_fit * p->rec->n_channels * n);
-        if (!J_polish)
-            rc = bs_error(err, BS_ERR_RUN, "out of memory for the Jacobian");
-        if (rc || (rc = polish(&e, params, n, best, &ssr, LM_MAX_STEPS,
-                               p->max_evals > 0 ? p->max_evals : 200, J_polish, &J_valid, err))) {
-            free(J_polish);
-            evaluator_free(&e);
-            cal_result_free(out);
-            return rc;
-        }
-    } else if (n > 0) {
+    int lm = p->method == CAL_LEVENBERG_MARQUARDT;
+    if (n > 0 && !lm) {
         nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)n);
         for (int k = 0; k < n; k++) {
             lo[k] = 0;
@@ -910,17 +907,20 @@ int calibrate_fit(const CalProblem *p, CalParam *params, int n, CalResult *out, 
             return BS_ERR_INPUT;
         }
         memcpy(best, o.best_values, sizeof(double) * n);
-        if (p->polish_steps > 0) {
-            double ssr = o.best;
-            J_polish = malloc(sizeof *J_polish * (size_t)e.n_fit * p->rec->n_channels * n);
-            if (!J_polish)
-                rc = bs_error(err, BS_ERR_RUN, "out of memory for the Jacobian");
-            if (rc || (rc = polish(&e, params, n, best, &ssr, p->polish_steps, INT_MAX, J_polish, &J_valid, err))) {
-                free(J_polish);
-                evaluator_free(&e);
-                cal_result_free(out);
-                return rc;
-            }
+    }
+    /* Levenberg-Marquardt: the whole fit (within max_evals), or the polish after BOBYQA */
+    int lm_steps = lm ? LM_MAX_STEPS : p->polish_steps;
+    if (n > 0 && lm_steps > 0) {
+        double ssr = o.best;
+        J_polish = malloc(sizeof *J_polish * (size_t)e.n_fit * p->rec->n_channels * n);
+        if (!J_polish)
+            rc = bs_error(err, BS_ERR_RUN, "out of memory for the Jacobian");
+        int max_sims = !lm ? INT_MAX : p->max_evals > 0 ? p->max_evals : 200;
+        if (rc || (rc = polish(&e, params, n, best, &ssr, lm_steps, max_sims, J_polish, &J_valid, err))) {
+            free(J_polish);
+            evaluator_free(&e);
+            cal_result_free(out);
+            return rc;
         }
     }
     rc = evaluate(&e, best, 1, NULL, &out->after, err);

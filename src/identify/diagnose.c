@@ -108,7 +108,6 @@ static CalProblem problem_with(const CalSetup *s, const State *st, const Fixed *
     p.fixed = f->ov;
     p.n_fixed = f->n;
     p.max_evals = opt->max_evals;
-    p.initial_step = 0.1;
     p.method = CAL_LEVENBERG_MARQUARDT; /* started near the optimum (the screen's step, the
                                            round's state): a few Jacobians */
     return p;
@@ -253,7 +252,6 @@ static int staged_fit(const CalSetup *s, const State *st, const CalProblem *p0, 
             return bs_error(err, BS_ERR_RUN, "out of memory");
         p.mask = m;
         p.skip_covariance = 1;
-        p.polish_steps = 0;
         p.max_evals = p0->max_evals / 2 > 8 ? p0->max_evals / 2 : 8;
         CalResult r;
         int rc = calibrate_fit(&p, params, n, &r, err);
@@ -547,7 +545,6 @@ static int fit_candidate(const CalSetup *s, const State *st, const DiagCandidate
     params_out[np].start = start;
     np++;
     *n_out = np;
-    p.polish_steps = 3; /* joint fits of a level and a damping law lie along a valley */
     if (np > 2)
         p.max_evals = opt->max_evals * np / 2; /* a joint fit needs more */
     return staged_fit(s, st, &p, params_out, np, res, err);
@@ -1212,7 +1209,6 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
         }
         pe.mask = m;
         pe.skip_covariance = 1;
-        pe.xtol = 3e-3;   /* a start for the whole window's fit */
         pe.max_evals = 8;
         rc = calibrate_fit(&pe, st.params, st.n_params, &base, err);
         free(m);
@@ -1255,10 +1251,7 @@ int diagnose_run(CalSetup *s, const DiagnoseOptions *opt_in, DiagnoseResult *res
         base.bic = cal_bic(e0.ssr_fit, e0.n_fit, st.n_params + s->rec.n_channels + (p.max_shift > 0));
     } else {
         cal_eval_free(&e0);
-        CalProblem pf = p;
-        if (early)
-            pf.initial_step = 0.01; /* from the first swings' values */
-        rc = calibrate_fit(&pf, st.params, st.n_params, &base, err);
+        rc = calibrate_fit(&p, st.params, st.n_params, &base, err);
         res->sims += base.n_evals;
         res->sims_align += base.n_evals;
         if (rc)
